@@ -1,0 +1,12 @@
+"""lerobot-unitachand: UniTacHand (Zhang et al., 2025) as a LeRobot 0.6.1 plugin.
+
+Importing this package has no side effect on LeRobot's registries; :func:`register` (called by the
+``lerobot_*_unitachand`` plugin distributions that LeRobot discovers) registers our processor steps.
+"""
+
+__version__ = "0.1.0"
+
+
+def register() -> None:
+    """Register UniTacHand's LeRobot processor steps (idempotent: modules register on first import)."""
+    from lerobot_unitachand import processor  # noqa: F401

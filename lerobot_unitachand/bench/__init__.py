@@ -1,0 +1,1 @@
+"""Benchmarks behind ``unitachand bench <name>``: one module per benchmark, each exposing ``add_parser``."""

@@ -1,0 +1,1 @@
+"""LeRobot processor steps (registered with ``ProcessorStepRegistry`` on import)."""
