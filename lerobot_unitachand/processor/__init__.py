@@ -1,1 +1,5 @@
-"""LeRobot processor steps (registered with ``ProcessorStepRegistry`` on import)."""
+"""LeRobot processor steps (registered with ``ProcessorStepRegistry`` when this package is imported)."""
+
+from lerobot_unitachand.processor.uv_projection import UVProjectionStep
+
+__all__ = ["UVProjectionStep"]
