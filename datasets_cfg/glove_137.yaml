@@ -7,548 +7,548 @@ sensors:
 - name: thumb_proximal_0_0
   region: thumb
   corners: [1056, 1058, 1070, 1068]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_proximal_0_1
   region: thumb
   corners: [1058, 1060, 1072, 1070]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_middle_0_0
   region: thumb
   corners: [1092, 1094, 1106, 1104]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_middle_0_1
   region: thumb
   corners: [1094, 1096, 1108, 1106]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_middle_1_0
   region: thumb
   corners: [1104, 1106, 1118, 1116]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_middle_1_1
   region: thumb
   corners: [1106, 1108, 1120, 1118]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_distal_0_0
   region: thumb
   corners: [1128, 1130, 1142, 1140]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_distal_0_1
   region: thumb
   corners: [1130, 1132, 1144, 1142]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_distal_1_0
   region: thumb
   corners: [1140, 1142, 1154, 1152]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_distal_1_1
   region: thumb
   corners: [1142, 1144, 1156, 1154]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_tip_0_0
   region: thumb
   corners: [1152, 1154, 1166, 1164]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: thumb_tip_0_1
   region: thumb
   corners: [1154, 1156, 1168, 1166]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_proximal_0_0
   region: index
   corners: [923, 925, 937, 935]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_proximal_0_1
   region: index
   corners: [925, 927, 939, 937]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_proximal_1_0
   region: index
   corners: [935, 937, 949, 947]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_proximal_1_1
   region: index
   corners: [937, 939, 951, 949]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_proximal_2_0
   region: index
   corners: [947, 949, 961, 959]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_proximal_2_1
   region: index
   corners: [949, 951, 963, 961]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_middle_0_0
   region: index
   corners: [971, 973, 985, 983]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_middle_0_1
   region: index
   corners: [973, 975, 987, 985]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_middle_1_0
   region: index
   corners: [983, 985, 997, 995]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_middle_1_1
   region: index
   corners: [985, 987, 999, 997]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_distal_0_0
   region: index
   corners: [1007, 1009, 1021, 1019]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_distal_0_1
   region: index
   corners: [1009, 1011, 1023, 1021]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_distal_1_0
   region: index
   corners: [1019, 1021, 1033, 1031]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_distal_1_1
   region: index
   corners: [1021, 1023, 1035, 1033]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_tip_0_0
   region: index
   corners: [1031, 1033, 1045, 1043]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: index_tip_0_1
   region: index
   corners: [1033, 1035, 1047, 1045]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_proximal_0_0
   region: middle
   corners: [790, 792, 804, 802]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_proximal_0_1
   region: middle
   corners: [792, 794, 806, 804]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_proximal_1_0
   region: middle
   corners: [802, 804, 816, 814]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_proximal_1_1
   region: middle
   corners: [804, 806, 818, 816]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_proximal_2_0
   region: middle
   corners: [814, 816, 828, 826]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_proximal_2_1
   region: middle
   corners: [816, 818, 830, 828]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_middle_0_0
   region: middle
   corners: [838, 840, 852, 850]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_middle_0_1
   region: middle
   corners: [840, 842, 854, 852]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_middle_1_0
   region: middle
   corners: [850, 852, 864, 862]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_middle_1_1
   region: middle
   corners: [852, 854, 866, 864]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_distal_0_0
   region: middle
   corners: [874, 876, 888, 886]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_distal_0_1
   region: middle
   corners: [876, 878, 890, 888]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_distal_1_0
   region: middle
   corners: [886, 888, 900, 898]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_distal_1_1
   region: middle
   corners: [888, 890, 902, 900]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_tip_0_0
   region: middle
   corners: [898, 900, 912, 910]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: middle_tip_0_1
   region: middle
   corners: [900, 902, 914, 912]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_proximal_0_0
   region: ring
   corners: [657, 659, 671, 669]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_proximal_0_1
   region: ring
   corners: [659, 661, 673, 671]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_proximal_1_0
   region: ring
   corners: [669, 671, 683, 681]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_proximal_1_1
   region: ring
   corners: [671, 673, 685, 683]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_proximal_2_0
   region: ring
   corners: [681, 683, 695, 693]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_proximal_2_1
   region: ring
   corners: [683, 685, 697, 695]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_middle_0_0
   region: ring
   corners: [705, 707, 719, 717]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_middle_0_1
   region: ring
   corners: [707, 709, 721, 719]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_middle_1_0
   region: ring
   corners: [717, 719, 731, 729]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_middle_1_1
   region: ring
   corners: [719, 721, 733, 731]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_distal_0_0
   region: ring
   corners: [741, 743, 755, 753]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_distal_0_1
   region: ring
   corners: [743, 745, 757, 755]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_distal_1_0
   region: ring
   corners: [753, 755, 767, 765]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_distal_1_1
   region: ring
   corners: [755, 757, 769, 767]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_tip_0_0
   region: ring
   corners: [765, 767, 779, 777]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: ring_tip_0_1
   region: ring
   corners: [767, 769, 781, 779]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_proximal_0_0
   region: pinky
   corners: [524, 526, 538, 536]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_proximal_0_1
   region: pinky
   corners: [526, 528, 540, 538]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_proximal_1_0
   region: pinky
   corners: [536, 538, 562, 560]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_proximal_1_1
   region: pinky
   corners: [538, 540, 564, 562]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_middle_0_0
   region: pinky
   corners: [572, 574, 598, 596]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_middle_0_1
   region: pinky
   corners: [574, 576, 600, 598]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_distal_0_0
   region: pinky
   corners: [608, 610, 622, 620]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_distal_0_1
   region: pinky
   corners: [610, 612, 624, 622]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_distal_1_0
   region: pinky
   corners: [620, 622, 634, 632]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_distal_1_1
   region: pinky
   corners: [622, 624, 636, 634]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_tip_0_0
   region: pinky
   corners: [632, 634, 646, 644]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: pinky_tip_0_1
   region: pinky
   corners: [634, 636, 648, 646]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_0
   region: palm
   corners: [2, 4, 100, 98]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_1
   region: palm
   corners: [4, 6, 102, 100]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_2
   region: palm
   corners: [6, 8, 104, 102]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_3
   region: palm
   corners: [8, 10, 106, 104]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_4
   region: palm
   corners: [10, 12, 108, 106]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_5
   region: palm
   corners: [12, 14, 110, 108]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_6
   region: palm
   corners: [14, 16, 112, 110]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_7
   region: palm
   corners: [16, 18, 114, 112]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_8
   region: palm
   corners: [18, 20, 116, 114]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_0_9
   region: palm
   corners: [20, 22, 118, 116]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_0
   region: palm
   corners: [98, 100, 193, 191]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_1
   region: palm
   corners: [100, 102, 195, 193]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_2
   region: palm
   corners: [102, 104, 197, 195]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_3
   region: palm
   corners: [104, 106, 199, 197]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_4
   region: palm
   corners: [106, 108, 201, 199]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_5
   region: palm
   corners: [108, 110, 203, 201]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_6
   region: palm
   corners: [110, 112, 205, 203]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_7
   region: palm
   corners: [112, 114, 207, 205]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_8
   region: palm
   corners: [114, 116, 209, 207]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_1_9
   region: palm
   corners: [116, 118, 211, 209]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_0
   region: palm
   corners: [191, 193, 289, 287]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_1
   region: palm
   corners: [193, 195, 291, 289]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_2
   region: palm
   corners: [195, 197, 293, 291]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_3
   region: palm
   corners: [197, 199, 295, 293]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_4
   region: palm
   corners: [199, 201, 297, 295]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_5
   region: palm
   corners: [201, 203, 299, 297]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_6
   region: palm
   corners: [203, 205, 301, 299]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_7
   region: palm
   corners: [205, 207, 303, 301]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_8
   region: palm
   corners: [207, 209, 305, 303]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_2_9
   region: palm
   corners: [209, 211, 307, 305]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_0
   region: palm
   corners: [287, 289, 385, 383]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_1
   region: palm
   corners: [289, 291, 387, 385]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_2
   region: palm
   corners: [291, 293, 389, 387]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_3
   region: palm
   corners: [293, 295, 391, 389]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_4
   region: palm
   corners: [295, 297, 393, 391]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_5
   region: palm
   corners: [297, 299, 395, 393]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_6
   region: palm
   corners: [299, 301, 397, 395]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_7
   region: palm
   corners: [301, 303, 399, 397]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_8
   region: palm
   corners: [303, 305, 401, 399]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_3_9
   region: palm
   corners: [305, 307, 403, 401]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_0
   region: palm
   corners: [383, 385, 481, 479]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_1
   region: palm
   corners: [385, 387, 483, 481]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_2
   region: palm
   corners: [387, 389, 485, 483]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_3
   region: palm
   corners: [389, 391, 487, 485]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_4
   region: palm
   corners: [391, 393, 489, 487]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_5
   region: palm
   corners: [393, 395, 491, 489]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_6
   region: palm
   corners: [395, 397, 493, 491]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_7
   region: palm
   corners: [397, 399, 495, 493]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_8
   region: palm
   corners: [399, 401, 497, 495]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: palm_4_9
   region: palm
   corners: [401, 403, 499, 497]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_thumb_cmc
   region: bend
   corners: [213, 118, 1060, 1056]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_thumb_mcp
   region: bend
   corners: [1080, 1084, 1096, 1092]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_thumb_ip
   region: bend
   corners: [1116, 1120, 1132, 1128]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_index_mcp
   region: bend
   corners: [496, 500, 927, 923]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_index_pip
   region: bend
   corners: [959, 963, 975, 971]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_index_dip
   region: bend
   corners: [995, 999, 1011, 1007]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_middle_mcp
   region: bend
   corners: [490, 494, 794, 790]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_middle_pip
   region: bend
   corners: [826, 830, 842, 838]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_middle_dip
   region: bend
   corners: [862, 866, 878, 874]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_ring_mcp
   region: bend
   corners: [484, 488, 661, 657]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_ring_pip
   region: bend
   corners: [693, 697, 709, 705]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_ring_dip
   region: bend
   corners: [729, 733, 745, 741]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_pinky_mcp
   region: bend
   corners: [478, 482, 528, 524]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_pinky_pip
   region: bend
   corners: [560, 564, 576, 572]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]
 - name: bend_pinky_dip
   region: bend
   corners: [596, 600, 612, 608]
-  calibration: [0.0, 4095.0]
+  calibration: [120.0, 3720.0]

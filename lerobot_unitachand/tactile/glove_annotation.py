@@ -36,7 +36,10 @@ BEND_ROWS = {"thumb": {"cmc": (0, 1), "mcp": (3, 4), "ip": (6, 7)}}
 BEND_ROWS.update({f: {"mcp": (0, 1), "pip": (4, 5), "dip": (7, 8)} for f in ("index", "middle", "ring", "pinky")})
 PALM_COLUMNS = [(2 + 2 * i, 4 + 2 * i) for i in range(10)]
 PALM_BANDS = [(2 * b, 2 * b + 2) for b in range(5)]
-DEFAULT_CALIBRATION = (0.0, 4095.0)
+# nominal calibration of the simulated glove (baseline, baseline + span; see sim.params.GloveSensorParams):
+# a lab replaces it per sensor from a rest recording and a full-press recording of its own glove
+DEFAULT_CALIBRATION = (120.0, 3720.0)
+VALUE_RANGE = (0.0, 4095.0)  # 12-bit ADC
 
 
 def _quad(ring0, ring1, j0, j1):
@@ -65,7 +68,7 @@ def annotate(hand: OpenHand | None = None) -> dict:
         rings = template.tube_rings[finger]
         for joint, (k0, k1) in joints.items():
             add(f"bend_{finger}_{joint}", "bend", _quad(rings[k0], rings[k1], *BEND_ACROSS))
-    return {"name": "unitachand-glove-137", "hand_id": OpenHand.hand_id, "value_range": list(DEFAULT_CALIBRATION),
+    return {"name": "unitachand-glove-137", "hand_id": OpenHand.hand_id, "value_range": list(VALUE_RANGE),
             "regions": list(GLOVE_REGIONS), "sensors": sensors}
 
 

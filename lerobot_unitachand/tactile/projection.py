@@ -108,7 +108,8 @@ class CompactCells:
         self.average = sp.csr_matrix((1.0 / counts[index[cell_of_texel[texels]]], (index[cell_of_texel[texels]], texels)),
                                      shape=(len(self.cells), res * res))
         self.grid = grid
-        self.matrices = {d: np.asarray((self.average @ op.matrix).todense(), dtype=np.float32) for d, op in operators.items()}
+        # each cell depends on a handful of sensors: sparse (D, N) operators, ~100x fewer MACs than dense
+        self.matrices = {d: (self.average @ op.matrix).tocsr().astype(np.float32) for d, op in operators.items()}
         self.masks = {d: np.asarray(self.average @ op.mask.ravel().astype(np.float64)).ravel() > 0 for d, op in operators.items()}
 
     @property
@@ -116,7 +117,10 @@ class CompactCells:
         return len(self.cells)
 
     def apply(self, domain: str, x: np.ndarray) -> np.ndarray:
-        return np.asarray(x, dtype=np.float32) @ self.matrices[domain].T
+        """(..., N) -> (..., D) float32."""
+        x = np.asarray(x, dtype=np.float32)
+        flat = x.reshape(-1, x.shape[-1])
+        return np.ascontiguousarray((self.matrices[domain] @ flat.T).T).reshape(*x.shape[:-1], self.dim)
 
     def to_image(self, vector: np.ndarray) -> np.ndarray:
         """(..., D) -> (..., grid, grid) image of the compact cells (NaN where no cell), for plots."""
