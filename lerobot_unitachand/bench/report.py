@@ -1,14 +1,13 @@
 """Printing benchmark results: a readable table by default, one JSON object with ``--json``."""
 
 import json
+import os
 import platform
 import sys
 
-import torch
-
 
 def machine() -> dict:
-    return {"python": platform.python_version(), "cpu_threads": torch.get_num_threads(), "platform": platform.platform()}
+    return {"python": platform.python_version(), "cpu_threads": len(os.sched_getaffinity(0)), "platform": platform.platform()}
 
 
 def emit(name: str, rows: list[dict], as_json: bool, extra: dict | None = None) -> None:
