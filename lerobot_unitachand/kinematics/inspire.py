@@ -227,21 +227,29 @@ class InspireHandModel:
         areas = np.concatenate([m.area_faces for _, m in meshes])
         self._triangle_p = areas / areas.sum()
 
-    def sample_surface(self, n: int, q6=None, seed: int = 0) -> np.ndarray:
-        """``n`` area-uniform points on the hand surface at pose ``q6`` (default open): (…, n, 3).
-
-        The same seed picks the same surface points (in link coordinates) for every pose, so a batch of
-        poses gives corresponding points.
-        """
+    def _surface_samples(self, n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+        """``n`` area-uniform points in link coordinates and their link indices (sorted by link)."""
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise ValueError(f"n: expected a positive int, got {n!r}")
         rng = np.random.default_rng(seed)
         tri = np.sort(rng.choice(len(self._triangles), size=n, p=self._triangle_p))  # sorted: links contiguous
         r1, r2 = np.sqrt(rng.random(n)), rng.random(n)
         weights = np.stack([1.0 - r1, r1 * (1.0 - r2), r1 * r2], axis=1)
-        local = np.einsum("nk,nkj->nj", weights, self._triangles[tri])
+        return np.einsum("nk,nkj->nj", weights, self._triangles[tri]), self._triangle_link[tri]
+
+    def sample_surface(self, n: int, q6=None, seed: int = 0) -> np.ndarray:
+        """``n`` area-uniform points on the hand surface at pose ``q6`` (default open): (…, n, 3).
+
+        The same seed picks the same surface points (in link coordinates) for every pose, so a batch of
+        poses gives corresponding points.
+        """
+        local, links = self._surface_samples(n, seed)
         rot, trans, batch = self._frames(q6)
-        return self._place(local, _runs(self._triangle_link[tri]), rot, trans).reshape(batch + (n, 3))
+        return self._place(local, _runs(links), rot, trans).reshape(batch + (n, 3))
+
+    def surface_sample_links(self, n: int, seed: int = 0) -> tuple[str, ...]:
+        """Link name of each point :meth:`sample_surface` returns for the same ``n`` and ``seed``."""
+        return tuple(self.link_names[i] for i in self._surface_samples(n, seed)[1])
 
     def surface_mesh(self, q6=None) -> trimesh.Trimesh:
         """The link boxes at one pose (6,) as one (unprocessed) mesh, for rendering and inspection."""
