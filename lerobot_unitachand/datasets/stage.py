@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lerobot_unitachand.datasets.writer import EpisodeRecord
+from lerobot_unitachand.datasets.record import EpisodeRecord
 
 _NAME = re.compile(r"^episode_(\d{6})$")
 

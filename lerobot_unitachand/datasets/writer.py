@@ -9,7 +9,6 @@ import logging
 import shutil
 from collections.abc import Iterable
 from contextlib import contextmanager, suppress
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import datasets as hf_datasets
@@ -19,6 +18,7 @@ from tqdm import tqdm
 
 from lerobot_unitachand import __version__
 from lerobot_unitachand.datasets.card import write_card
+from lerobot_unitachand.datasets.record import EpisodeRecord  # noqa: F401 - the writer's input type, re-exported
 from lerobot_unitachand.datasets.meta import FORMAT, FORMAT_VERSION, copy_layouts, write_meta
 from lerobot_unitachand.datasets.schema import DTYPES, build_features, derive_missing, load_schema, validate_episode
 from lerobot_unitachand.tactile.canonical import TactileProjector
@@ -27,17 +27,6 @@ log = logging.getLogger(__name__)
 SPLITS = ("train", "val")
 RESERVED_META = ("format", "format_version", "kind", "fps", "repo_id", "package_version", "projection", "episodes",
                  "split", "objects")
-
-
-@dataclass
-class EpisodeRecord:
-    """One episode: ``frames`` maps feature keys to (T, ...) arrays; ``meta`` is JSON provenance (object,
-    category, grasp type, subject, seed, ``split`` "train"/"val" ...). Derivable features may be left out
-    (``observation.glove.pose``, ``observation.uv.*``, ``observation.domain``)."""
-
-    frames: dict[str, np.ndarray]
-    task: str
-    meta: dict = field(default_factory=dict)
 
 
 def partial_path(root: str | Path) -> Path:

@@ -61,14 +61,12 @@ class HandModel:
     def forward(self, betas=None, thetas=None, batch_size: int | None = None) -> HandOutput:
         """Shape and pose the hand. ``betas`` (B,10) and ``thetas`` (B,48) accept numpy or torch; missing = 0."""
         betas, thetas = _as_batch(betas, N_BETAS, "betas", batch_size), _as_batch(thetas, N_THETAS, "thetas", batch_size)
-        if betas.shape[0] != thetas.shape[0]:
-            if betas.shape[0] == 1:
-                betas = betas.expand(thetas.shape[0], -1)
-            elif thetas.shape[0] == 1:
-                thetas = thetas.expand(betas.shape[0], -1)
-            else:
-                raise ValueError(f"betas batch {betas.shape[0]} and thetas batch {thetas.shape[0]} differ")
-        vertices, joints = self.shaped_rest(betas)
+        if betas.shape[0] not in (1, thetas.shape[0]) and thetas.shape[0] != 1:
+            raise ValueError(f"betas batch {betas.shape[0]} and thetas batch {thetas.shape[0]} differ")
+        vertices, joints = self.shaped_rest(betas)  # one shape for many poses is shaped once
+        batch = max(betas.shape[0], thetas.shape[0])
+        vertices, joints = vertices.expand(batch, -1, -1), joints.expand(batch, -1, -1)
+        thetas = thetas.expand(batch, -1)
         if (offsets := self.pose_offsets(thetas)) is not None:
             vertices = vertices + offsets
         posed, posed_joints, _ = skin(vertices, joints, thetas, self.weights.to(vertices.dtype), MANO_PARENTS)

@@ -253,6 +253,11 @@ class ObjectLibrary:
             raise KeyError(f"unknown set {set_name!r}; the library has {sorted(self.sets)}")
         return [self.objects[n] for n in self.sets[set_name] if n != EMPTY]
 
+    def object_id(self, name: str) -> int:
+        """A stable integer id: the object's position in the library file."""
+        self.get(name)
+        return list(self.objects).index(name)
+
     def bottle_pairs(self) -> list[tuple[SimObject, SimObject]]:
         """The bottles set as (empty, full) pairs."""
         bottles = self.subset("bottles")

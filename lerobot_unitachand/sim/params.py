@@ -6,8 +6,8 @@ object's (its contact stiffness in N/m spread over ``stiffness_area``). So a sof
 low-pressure contact and a hard one a small, sharp one for the same grip force, and what a hand feels
 depends on where its own surface meets the object.
 
-Sensors turn pressure into device counts: the glove's fabric sensors respond to the force on their
-rectangle, saturating (1 - exp(-F/F_sat)), with per-sensor baseline, span and sensitivity spread, crosstalk
+Sensors turn pressure into device counts: the glove's fabric sensors respond to the mean pressure on their
+rectangle, saturating (1 - exp(-P/P_sat)), with per-sensor baseline, span and sensitivity spread, crosstalk
 from adjacent sensors, read noise and a few dead sensors; the Inspire's taxels respond linearly to
 pressure with their own gain spread, noise, and dead taxels, clipped at 12 bits. Each simulated device
 instance draws its spreads from a seed.
@@ -32,7 +32,7 @@ class GloveSensorParams:
     baseline_spread: float = 40.0
     span_mean: float = 3600.0  # counts from rest to saturation
     span_spread: float = 250.0
-    saturation_force: float = 4.0  # N at which the response reaches 63 %
+    saturation_pressure: float = 20e3  # Pa at which the response reaches 63 % (piezoresistive fabric)
     sensitivity_spread: float = 0.15  # relative, per sensor
     crosstalk: float = 0.06  # fraction of the adjacent sensors' mean response added
     noise: float = 12.0  # counts, Gaussian

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lerobot_unitachand.sim import sdf
+from lerobot_unitachand.sim.contact import load
 from lerobot_unitachand.sim.hands import HumanHand, RobotHand
 from lerobot_unitachand.tactile.canonical import TactileProjector
 
@@ -40,14 +41,14 @@ def _pose(spot: np.ndarray, height: float, axis_x: bool) -> np.ndarray:
     return pose
 
 
-def _press(reading, spot, scenario: PressScenario, iterations: int = 30):
-    """Lower the shape onto ``spot`` until the normal force is ``scenario.force``; returns per-sensor pressure."""
+def _press(hand, skin, spot, scenario: PressScenario, iterations: int = 30) -> np.ndarray:
+    """Lower the shape onto ``spot`` until the normal load is ``scenario.force``; returns per-sensor pressure."""
     lo, hi = -0.05, 0.12  # heights of the shape's centre above the spot: deep contact .. none
     for _ in range(iterations):
         mid = (lo + hi) / 2
-        force = reading(_pose(spot, mid, scenario.axis_x))[0].normal_force
-        lo, hi = (mid, hi) if force > scenario.force else (lo, mid)
-    return reading(_pose(spot, hi, scenario.axis_x))
+        point_pressure, _ = hand.pressure(skin, scenario.shape, _pose(spot, mid, scenario.axis_x), scenario.stiffness)
+        lo, hi = (mid, hi) if load(point_pressure, skin.areas)[0] > scenario.force else (lo, mid)
+    return hand.pressure(skin, scenario.shape, _pose(spot, hi, scenario.axis_x), scenario.stiffness)[1][0]
 
 
 def press_frames(projector: TactileProjector, scenarios=SCENARIOS, seed: int = 0) -> dict[str, np.ndarray]:
@@ -60,10 +61,8 @@ def press_frames(projector: TactileProjector, scenarios=SCENARIOS, seed: int = 0
     robot_kp = projector.robot.keypoints(q)
     glove, taxels = [], []
     for s in scenarios:
-        _, pressure = _press(lambda pose: human.pressure(human_skin, s.shape.sdf, pose, s.stiffness), human_kp[list(s.spot)].mean(0), s)
-        glove.append(human.device.read(pressure, rng))
-        _, pressure = _press(lambda pose: robot.pressure(robot_skin, s.shape.sdf, pose, s.stiffness), robot_kp[list(s.spot)].mean(0), s)
-        taxels.append(robot.device.read(pressure, rng))
+        glove.append(human.device.read(_press(human, human_skin, human_kp[list(s.spot)].mean(0), s), rng))
+        taxels.append(robot.device.read(_press(robot, robot_skin, robot_kp[list(s.spot)].mean(0), s), rng))
     k = len(scenarios)
     return {"names": np.array([s.name for s in scenarios]), "glove_raw": np.array(glove), "inspire_raw": np.array(taxels),
             "hand_betas": np.zeros((k, 10)), "hand_theta": np.zeros((k, 48)), "inspire_q": np.zeros((k, 6))}

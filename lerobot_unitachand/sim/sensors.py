@@ -8,11 +8,10 @@ from lerobot_unitachand.sim.params import GloveSensorParams, InspireSensorParams
 class GloveDevice:
     """One glove instance: per-sensor baseline, span, sensitivity, dead sensors drawn from ``seed``."""
 
-    def __init__(self, sensor_areas: np.ndarray, corners: np.ndarray, params: GloveSensorParams = GloveSensorParams(), seed: int = 0):
+    def __init__(self, corners: np.ndarray, params: GloveSensorParams = GloveSensorParams(), seed: int = 0):
         rng = np.random.default_rng(seed)
-        n = len(sensor_areas)
+        n = len(corners)
         self.params = params
-        self.areas = np.asarray(sensor_areas, dtype=np.float64)
         self.baseline = np.clip(rng.normal(params.baseline_mean, params.baseline_spread, n), 0, None)
         self.span = rng.normal(params.span_mean, params.span_spread, n)
         self.sensitivity = np.clip(rng.normal(1.0, params.sensitivity_spread, n), 0.3, None)
@@ -22,8 +21,7 @@ class GloveDevice:
     def read(self, pressure: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """(..., N) Pa -> (..., N) raw counts (float, integer-valued, in [0, adc_max])."""
         p = self.params
-        force = pressure * self.areas * self.sensitivity
-        response = 1.0 - np.exp(-force / p.saturation_force)
+        response = 1.0 - np.exp(-pressure * self.sensitivity / p.saturation_pressure)
         response = response + p.crosstalk * (response @ self.adjacency.T)
         counts = self.baseline + self.span * np.clip(response, 0.0, 1.0)
         counts = np.where(self.dead, self.baseline, counts + rng.normal(0.0, p.noise, counts.shape))
