@@ -50,8 +50,8 @@ def test_one_inspire_patch_lands_on_the_matching_canonical_segment(projector):
 
 def test_projection_is_linear_masked_and_in_unit_range(projector):
     rng = np.random.default_rng(0)
-    for domain, n in (("glove", 137), ("inspire", 1062)):
-        a, b = rng.uniform(0, 4095, n), rng.uniform(0, 4095, n)
+    for domain, n, (lo, hi) in (("glove", 137, (120, 3720)), ("inspire", 1062, (0, 4095))):
+        a, b = rng.uniform(lo, hi, n), rng.uniform(lo, hi, n)  # inside the calibration: no clipping
         ua, ub, uab = (projector.map(domain, x, 64) for x in (a, b, (a + b) / 2))
         np.testing.assert_allclose(uab, (ua + ub) / 2, atol=1e-5)
         mask = projector.space.mask(domain, 64)
