@@ -15,6 +15,7 @@ import torch
 
 from lerobot_unitachand.hand.base import FINGER_JOINTS, FINGERS, OPENPOSE_FROM_MANO, HandModel
 from lerobot_unitachand.hand.lbs import MANO_PARENTS, axis_angle_to_matrix, kinematic_chain
+from lerobot_unitachand.hand.rotations import axis_angle, kabsch, swing
 from lerobot_unitachand.utils.threads import single_threaded
 
 PALM_KEYPOINTS = (0, 5, 9, 13, 17)  # wrist and the four finger MCPs
@@ -43,58 +44,20 @@ class KeypointModel:
         return torch.cat([posed, tips], 1)[:, list(OPENPOSE_FROM_MANO)]
 
 
-def _kabsch(source: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """Rotation R minimising |R (source - mean) - (target - mean)|."""
-    h = (source - source.mean(0)).T @ (target - target.mean(0))
-    u, _, vt = np.linalg.svd(h)
-    d = np.sign(np.linalg.det(vt.T @ u.T))
-    return vt.T @ np.diag([1.0, 1.0, d]) @ u.T
-
-
-def _swing(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Smallest rotation taking direction a onto direction b."""
-    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
-    axis = np.cross(a, b)
-    s, c = np.linalg.norm(axis), float(a @ b)
-    if s < 1e-9:
-        if c > 0:
-            return np.eye(3)
-        perp = np.cross(a, [1.0, 0, 0] if abs(a[0]) < 0.9 else [0, 1.0, 0])  # 180°: any axis normal to a
-        axis, s = perp / np.linalg.norm(perp), 0.0
-        return _rotation(axis, np.pi)
-    return _rotation(axis / s, np.arctan2(s, c))
-
-
-def _rotation(axis, angle):
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
-
-
-def _axis_angle(rot: np.ndarray) -> np.ndarray:
-    angle = np.arccos(np.clip((np.trace(rot) - 1) / 2, -1.0, 1.0))
-    if angle < 1e-8:
-        return np.zeros(3)
-    axis = np.array([rot[2, 1] - rot[1, 2], rot[0, 2] - rot[2, 0], rot[1, 0] - rot[0, 1]])
-    if np.sin(angle) < 1e-6:  # ~180°: axis from the symmetric part
-        axis = np.sqrt(np.clip((np.diag(rot) + 1) / 2, 0, None)) * np.sign(axis + 1e-12)
-        return axis / np.linalg.norm(axis) * angle
-    return axis / (2 * np.sin(angle)) * angle
-
-
 def closed_form_pose(model: KeypointModel, keypoints: np.ndarray) -> np.ndarray:
     """θ (48,) aligning the model's bones with the directions of ``keypoints`` (21,3)."""
     rest = model.rest
     theta = np.zeros((16, 3))
-    root = _kabsch(rest[list(PALM_KEYPOINTS)], keypoints[list(PALM_KEYPOINTS)])
-    theta[0] = _axis_angle(root)
+    root = kabsch(rest[list(PALM_KEYPOINTS)], keypoints[list(PALM_KEYPOINTS)])
+    theta[0] = axis_angle(root)
     for k, finger in enumerate(FINGERS):
         kp = [1 + 4 * k + i for i in range(4)]  # base joint .. tip in OpenPose order
         parent_global = root
         for n, joint in enumerate(FINGER_JOINTS[finger]):
             rest_dir = parent_global @ (rest[kp[n + 1]] - rest[kp[n]])
             target_dir = keypoints[kp[n + 1]] - keypoints[kp[n]]
-            global_rot = _swing(rest_dir, target_dir) @ parent_global
-            theta[joint] = _axis_angle(parent_global.T @ global_rot)
+            global_rot = swing(rest_dir, target_dir) @ parent_global
+            theta[joint] = axis_angle(parent_global.T @ global_rot)
             parent_global = global_rot
     return theta.ravel()
 
