@@ -2,9 +2,16 @@
 
 Real devices add their own turnaround: the Inspire hand is expected at 10–30 full tactile sweeps/s, a
 RealMan state query at a few ms. These numbers bound what the drivers themselves cost.
+
+The last row is the sustained stock ``lerobot-record`` loop with ``realman_inspire`` (1086 state values),
+the glove teleoperator and one 640×480 ``unitachand_sim`` camera at 40 Hz, video encoded while recording:
+frames per second of episode, and the loop interval read back from the camera frames' own indices (one
+camera period per frame when nothing is skipped or repeated).
 """
 
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -15,6 +22,8 @@ def add_parser(subparsers) -> None:
     parser = subparsers.add_parser("drivers", help="Inspire / RealMan drivers against their loopback emulators")
     parser.add_argument("--json", action="store_true", help="one JSON object instead of a table")
     parser.add_argument("--seconds", type=float, default=1.0, help="time per measurement")
+    parser.add_argument("--record-seconds", type=float, default=10.0,
+                        help="length of the lerobot-record episode with one 640x480 camera (0: skip it)")
     parser.set_defaults(func=run)
 
 
@@ -68,6 +77,38 @@ def _arm_rows(seconds: float) -> list[dict]:
         return rows
 
 
+RECORD_FPS = 40
+
+
+def _record_rows(seconds: float) -> tuple[list[dict], dict]:
+    import av
+
+    from lerobot_robot_unitachand.loopback import Loopback, run_lerobot
+    from lerobot_robot_unitachand.sim_camera import frame_index
+    from lerobot_unitachand.emulators.scene import scene
+
+    with tempfile.TemporaryDirectory() as tmp, Loopback(scene(["ball"])) as rig:
+        root = Path(tmp) / "bench"
+        result = run_lerobot("record", [
+            *rig.robot_flags(), *rig.teleop_flags(),
+            f"--robot.cameras={{front: {{type: unitachand_sim, width: 640, height: 480, fps: {RECORD_FPS}}}}}",
+            "--dataset.repo_id=local/bench", f"--dataset.root={root}", "--dataset.single_task=bench",
+            f"--dataset.fps={RECORD_FPS}", "--dataset.num_episodes=1", f"--dataset.episode_time_s={seconds}",
+            "--dataset.reset_time_s=0", "--dataset.video=true", "--dataset.streaming_encoding=true",
+            "--dataset.encoder_threads=1", "--dataset.push_to_hub=false", "--play_sounds=false"], Path(tmp))
+        if result.returncode:
+            raise RuntimeError(f"lerobot-record failed: {result.stderr[-2000:]}")
+        with av.open(str(next(root.glob("videos/observation.images.front/*/*.mp4")))) as video:
+            indices = np.array([frame_index(f.to_ndarray(format="rgb24")) for f in video.decode(video=0)])
+    steps = np.diff(indices) % 2**16  # camera periods between consecutive recorded frames
+    slow = sum("Record loop is running slower" in line for line in result.stderr.splitlines())
+    row = _row(f"lerobot-record at {RECORD_FPS} Hz, 1 camera 640x480 (frames/s of episode; loop interval)",
+               (steps / RECORD_FPS).tolist())
+    row.update(n=len(indices), per_s=len(indices) / seconds)
+    return [row], {"record_camera_frames_skipped": int(np.maximum(steps - 1, 0).sum()),
+                   "record_camera_frames_repeated": int((steps == 0).sum()), "record_slow_loop_warnings": slow}
+
+
 def _free_udp_port() -> int:
     import socket
 
@@ -78,5 +119,10 @@ def _free_udp_port() -> int:
 
 def run(args) -> int:
     rows = _hand_rows(args.seconds) + _arm_rows(args.seconds)
-    emit("drivers", rows, args.json, {"note": "loopback emulators; per_s = calls per second, p50/p95 per call"})
+    extra = {"note": "loopback emulators; per_s = calls per second, p50/p95 per call"}
+    if args.record_seconds > 0:
+        record_rows, record_extra = _record_rows(args.record_seconds)
+        rows += record_rows
+        extra.update(record_extra)
+    emit("drivers", rows, args.json, extra)
     return 0

@@ -14,6 +14,9 @@ def add_parser(subparsers) -> None:
     inspire = devices.add_parser("inspire", help="Inspire RH56DFTP hand over Modbus TCP")
     inspire.add_argument("--host", default="127.0.0.1")
     inspire.add_argument("--port", type=int, default=6000)
+    inspire.add_argument("--scene", help="simulated touch: a preset (ball, bar, none) or several, comma-separated, "
+                         "shown --scene-period s each; default: no touch")
+    inspire.add_argument("--scene-period", type=float, help="seconds each object of a multi-object scene is shown")
     inspire.set_defaults(func=_inspire)
 
     realman = devices.add_parser("realman", help="RealMan arm controller (JSON over TCP + UDP state push)")
@@ -27,7 +30,10 @@ def add_parser(subparsers) -> None:
     glove.add_argument("--host", default="127.0.0.1", help="receiver address")
     glove.add_argument("--port", type=int, default=9870, help="receiver port")
     glove.add_argument("--rate", type=float, default=40.0, help="frames per second")
-    glove.add_argument("--file", help="npz recording (t, keypoints, wrist_pose, pressures); default: a synthetic grasp")
+    source = glove.add_mutually_exclusive_group()
+    source.add_argument("--file", help="npz recording (t, keypoints, wrist_pose, pressures); "
+                        "default: a synthetic grasp")
+    source.add_argument("--presses", action="store_true", help="simulated presses into the flat hand (sim.samples)")
     glove.set_defaults(func=_glove)
 
 
@@ -45,8 +51,14 @@ def _run_until_interrupted(device, describe) -> int:
 def _inspire(args) -> int:
     from lerobot_unitachand.emulators.inspire_server import InspireEmulator
 
-    emulator = InspireEmulator(args.host, args.port)
-    return _run_until_interrupted(emulator, lambda: "Inspire RH56DFTP emulator: Modbus TCP on %s:%d" % emulator.address)
+    touch = None
+    if args.scene:
+        from lerobot_unitachand.emulators.scene import scene
+
+        touch = scene(args.scene.split(","), args.scene_period)
+    emulator = InspireEmulator(args.host, args.port, touch_source=touch)
+    return _run_until_interrupted(emulator, lambda: "Inspire RH56DFTP emulator: Modbus TCP on %s:%d" % emulator.address
+                                  + (f", touch: {args.scene}" if args.scene else ""))
 
 
 def _realman(args) -> int:
@@ -61,8 +73,13 @@ def _glove(args) -> int:
     from lerobot_unitachand.drivers.glove_stream import load_npz
     from lerobot_unitachand.emulators.glove_sender import GloveSender, synthetic_frames
 
-    frames = load_npz(args.file) if args.file else synthetic_frames(rate_hz=args.rate)
+    if args.presses:
+        from lerobot_unitachand.emulators.scene import press_glove_frames
+
+        frames, source = press_glove_frames(rate_hz=args.rate), "simulated presses"
+    else:
+        frames = load_npz(args.file) if args.file else synthetic_frames(rate_hz=args.rate)
+        source = args.file or "synthetic grasp"
     sender = GloveSender(frames, args.host, args.port, rate_hz=args.rate)
-    source = args.file or "synthetic grasp"
     return _run_until_interrupted(sender, lambda: f"glove sender: {len(frames)} frames ({source}) over UDP-JSON to "
                                   f"{args.host}:{args.port} at {args.rate:g} Hz")
