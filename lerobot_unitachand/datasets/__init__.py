@@ -13,6 +13,7 @@ _EXPORTS = {
     "build_card": "card", "write_card": "card",
     "convert_recorded": "convert", "default_name_map": "convert",
     "push_dataset": "hub",
+    "mix_datasets": "mix",
     "FORMAT_VERSION": "meta", "KINDS": "meta", "dataset_projection_config": "meta", "read_meta": "meta",
     "check_projection": "reader", "load_paired_arrays": "reader", "open_unitachand": "reader", "read_columns": "reader",
     "build_features": "schema", "load_schema": "schema", "pose_from_keypoints": "schema", "validate_episode": "schema",

@@ -57,6 +57,7 @@ def _description(meta: dict, features: dict, total_frames: int) -> str:
         f"- **Splits:** {splits}",
         f"- **Projection:** hand `{proj['hand_id']}`, compact UV dimension D = {proj['compact_dim']}, "
         f"fingerprint `{proj['fingerprint']}` (layouts copied in `meta/unitachand/`)",
+        *([f"- **Mix:** {meta['mix']['summary']}"] if "mix" in meta else []),
         "",
         "### Tactile schema",
         "",

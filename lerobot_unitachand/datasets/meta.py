@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 from lerobot_unitachand.paths import cfg_file
-from lerobot_unitachand.tactile.canonical import ProjectionConfig, TactileProjector
+from lerobot_unitachand.tactile.canonical import ProjectionConfig, TactileProjector, get_projector
 from lerobot_unitachand.tactile.glove_layout import DEFAULT_GLOVE_LAYOUT
 from lerobot_unitachand.tactile.inspire_layout import LAYOUT_FILE
 from lerobot_unitachand.tactile.shape_fit import DEFAULT_SHAPE_FIT
@@ -22,7 +22,7 @@ LAYOUT_DIR = "meta/unitachand"
 LAYOUT_FILES = {"glove_layout": ("glove_layout.yaml", DEFAULT_GLOVE_LAYOUT),
                 "inspire_layout": ("inspire_layout.yaml", LAYOUT_FILE),
                 "shape_fit": ("shape_fit.json", DEFAULT_SHAPE_FIT)}
-KINDS = ("paired", "human", "robot")
+KINDS = ("paired", "human", "robot", "mixed")
 
 
 def copy_layouts(root: Path, projector: TactileProjector) -> None:
@@ -40,6 +40,14 @@ def dataset_projection_config(root: str | Path) -> ProjectionConfig:
     recorded = read_meta(root)["projection"]["projection_config"]
     paths = {field: str(root / LAYOUT_DIR / name) for field, (name, _) in LAYOUT_FILES.items()}
     return ProjectionConfig.from_dict({**recorded, **paths})
+
+
+def portable_projection_config(root: str | Path) -> ProjectionConfig:
+    """The shipped projection when it projects like the dataset did (nothing tied to the dataset's folder),
+    else :func:`dataset_projection_config`. For what outlives the dataset: policies, derived datasets."""
+    if get_projector().metadata()["fingerprint"] == read_meta(root)["projection"]["fingerprint"]:
+        return ProjectionConfig()
+    return dataset_projection_config(root)
 
 
 def write_meta(root: Path, meta: dict) -> None:

@@ -147,7 +147,7 @@ def derive_missing(kind: str, frames: dict[str, np.ndarray], projector: TactileP
     """Add the features that are functions of others when the caller left them out (never overwrites)."""
     schema = load_schema(kind)
     frames = dict(frames)
-    if "observation.domain" in schema.features:
+    if "observation.domain" in schema.features and schema.domain is not None:  # None: per frame (mixed)
         n = len(next(iter(frames.values()))) if frames else 0
         domain = frames.setdefault("observation.domain", np.full((n, 1), schema.domain, dtype=np.int64))
         if np.any(np.asarray(domain) != schema.domain):

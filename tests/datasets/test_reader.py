@@ -31,7 +31,7 @@ def _copy(written, kind, tmp_path, edit=None):
 @pytest.mark.parametrize(("edit", "kind", "message"), [
     (lambda m: m.update(format_version=2), None, r"format_version: expected 1 \(this lerobot-unitachand\), got 2"),
     (lambda m: m.update(format="other"), None, r"format: expected 'unitachand', got 'other'"),
-    (lambda m: m.update(kind="tactile"), None, r"kind: expected one of \['paired', 'human', 'robot'\], got 'tactile'"),
+    (lambda m: m.update(kind="tactile"), None, r"kind: expected one of \['paired', 'human', 'robot', 'mixed'\], got 'tactile'"),
     (None, "paired", r"expected a 'paired' dataset, got kind 'human'"),
 ])
 def test_open_refuses_bad_meta(edit, kind, message, written, tmp_path):

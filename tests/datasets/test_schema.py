@@ -64,7 +64,7 @@ def test_cameras(projector):
 
 
 @pytest.mark.parametrize(("kind", "kwargs", "message"), [
-    ("tactile", {}, r"kind: expected one of \['paired', 'human', 'robot'\], got 'tactile'"),
+    ("tactile", {}, r"kind: expected one of \['paired', 'human', 'robot', 'mixed'\], got 'tactile'"),
     ("paired", {"state_names": ["a"]}, r"state_names: kind 'paired' fixes these names itself"),
     ("paired", {"cameras": {"c": {"shape": (8, 8, 3)}}}, r"cameras: kind 'paired' has no cameras, got \['c'\]"),
     ("human", {"action_names": ["a"]}, r"state_names: the 'observation.state' feature needs its names"),

@@ -1,0 +1,5 @@
+"""Pre/post-processors of ``unitachand_act``: the shared tactile pipelines, under the name LeRobot looks up."""
+
+from .tactile_processor import make_tactile_pre_post_processors as make_unitachand_act_pre_post_processors
+
+__all__ = ["make_unitachand_act_pre_post_processors"]
