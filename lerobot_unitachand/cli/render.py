@@ -38,8 +38,8 @@ def run(args) -> int:
         q = frames["inspire_q"][k]
         robot_mesh = projector.robot.surface_mesh(q)
         taxels = projector.robot.taxels(q)
-        robot_vertices = human.vertices(projector.betas, projector.shape_fit.theta_ref)
-        written.append(save_hands(out / f"frame{k}_hands.png", projector.hand, human.vertices(frames["hand_betas"][k], frames["hand_theta"][k]),
+        robot_vertices = human.vertices(projector.betas, projector.shape_fit.theta_ref)[0]
+        written.append(save_hands(out / f"frame{k}_hands.png", projector.hand, human.vertices(frames["hand_betas"][k], frames["hand_theta"][k])[0],
                                   glove_map, robot_vertices, robot_map, robot_mesh, taxels.corners,
                                   projector.normalize("inspire", frames["inspire_raw"][k]) * 3, str(name)))
     for path in written:
