@@ -7,17 +7,25 @@ Everything works on in-memory tensors (:class:`PairedTensors`) and plain structu
 the module).
 """
 
-from lerobot_unitachand.alignment.artifact import Encoder, load_encoder, push_encoder_to_hub, save_encoder
-from lerobot_unitachand.alignment.augment import PairAugmenter
-from lerobot_unitachand.alignment.config import AlignConfig, AugConfig, LossConfig, ModelConfig
-from lerobot_unitachand.alignment.data import AlignStructure, PairedTensors
-from lerobot_unitachand.alignment.losses import alignment_losses, info_nce
-from lerobot_unitachand.alignment.model import AlignOutputs, Encoded, UniTacHandAligner
-from lerobot_unitachand.alignment.retrieval import retrieval_metrics
-from lerobot_unitachand.alignment.train import NonFiniteLossError, TrainResult
+import importlib
 
-__all__ = [
-    "AlignConfig", "AlignOutputs", "AlignStructure", "AugConfig", "Encoded", "Encoder", "LossConfig", "ModelConfig",
-    "NonFiniteLossError", "PairAugmenter", "PairedTensors", "TrainResult", "UniTacHandAligner", "alignment_losses",
-    "info_nce", "load_encoder", "push_encoder_to_hub", "retrieval_metrics", "save_encoder",
-]
+# public name -> submodule; imported on first use, so that ``alignment.config`` (the CLI's option list) does
+# not pull in torch
+_EXPORTS = {
+    "artifact": ["Encoder", "load_encoder", "push_encoder_to_hub", "save_encoder"],
+    "augment": ["PairAugmenter"],
+    "config": ["AlignConfig", "AugConfig", "LossConfig", "ModelConfig"],
+    "data": ["AlignStructure", "PairedTensors"],
+    "losses": ["alignment_losses", "info_nce"],
+    "model": ["AlignOutputs", "Encoded", "UniTacHandAligner"],
+    "retrieval": ["retrieval_metrics"],
+    "train": ["NonFiniteLossError", "TrainResult"],
+}
+_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
+__all__ = sorted(_MODULE_OF)
+
+
+def __getattr__(name: str):
+    if name not in _MODULE_OF:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(f"{__name__}.{_MODULE_OF[name]}"), name)

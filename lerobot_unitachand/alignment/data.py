@@ -181,5 +181,14 @@ class PairedTensors:
             moved[f.name] = x
         return PairedTensors(**moved)
 
+    def subset(self, idx: torch.Tensor) -> "PairedTensors":
+        """The frames ``idx`` (masks, structure and meta shared), e.g. a smaller paired-data budget."""
+        n = self.glove.shape[0]
+        picked = {f.name: getattr(self, f.name) for f in fields(self)}
+        for name, x in picked.items():
+            if isinstance(x, torch.Tensor) and x.dim() and x.shape[0] == n and not name.startswith("uv_mask"):
+                picked[name] = x.index_select(0, idx.to(x.device))
+        return PairedTensors(**picked)
+
     def take(self, idx: torch.Tensor, names: list[str]) -> dict[str, torch.Tensor]:
         return {name: getattr(self, name).index_select(0, idx) for name in names}

@@ -4,11 +4,20 @@ validation on the ``is_val`` split, checkpoints, exact resume, a JSON-lines log.
 Resuming is exact: the epoch's frame order is a pure function of (seed, epoch), and the augmentation and
 torch RNG states are checkpointed, so an interrupted-and-resumed run ends with the same weights as an
 uninterrupted one. Ctrl-C is deferred to the end of the current step, which is then checkpointed.
+
+Several processes (``accelerate launch``, one per GPU): the model and optimiser go through
+``Accelerator.prepare`` (DDP), ``batch_size`` stays the *global* batch, and each process trains on its share of
+every batch. There is no DataLoader: the frames already sit on each device, and every process draws the same
+global batch and augmentation (same seed and RNG state), so checkpoints hold one RNG state and resuming stays
+exact. InfoNCE sees the whole global batch: each process gathers the other processes' embeddings (without
+gradient) around its own, and its contrastive term is scaled by the process count so that DDP's gradient
+average equals the single-process gradient. One process keeps the plain loop, untouched.
 """
 
 import json
 import logging
 import math
+import os
 import signal
 import threading
 from contextlib import contextmanager
@@ -17,6 +26,8 @@ from pathlib import Path
 
 import draccus
 import torch
+import torch.distributed as dist
+import torch.nn.functional as F
 from tqdm import tqdm
 
 from lerobot_unitachand.alignment.artifact import first_difference, load_encoder
@@ -51,13 +62,23 @@ class TrainResult:
     encoder_dir: Path  # checkpoints/last/pretrained_model
 
 
+def _accelerator():
+    """An ``accelerate.Accelerator`` when launched on several processes, else None (the single-process path)."""
+    if int(os.environ.get("WORLD_SIZE", "1")) < 2:
+        return None
+    from accelerate import Accelerator
+
+    return Accelerator()
+
+
 class _Run:
     """State of one training run: data on the device, model, optimiser, RNGs, split indices."""
 
-    def __init__(self, cfg: AlignConfig, data: PairedTensors):
+    def __init__(self, cfg: AlignConfig, data: PairedTensors, accelerator=None):
         data.validate(cfg.model)
         self.cfg = cfg
-        self.device = torch.device(cfg.device)
+        self.accelerator = accelerator
+        self.device = accelerator.device if accelerator else torch.device(cfg.device)
         self.data = data.to(self.device)
         torch.manual_seed(cfg.seed)
         self.model = UniTacHandAligner(cfg.model, data.structure).to(self.device)
@@ -73,6 +94,26 @@ class _Run:
         self.steps_per_epoch = math.ceil(len(self.train_idx) / self.batch_size)
         self.positions = frame_positions(self.data.trajectory)
         self._perm: tuple[int, torch.Tensor] | None = None
+        self.forward = self.model  # the DDP wrapper once distributed
+        self.is_main = accelerator is None or accelerator.is_main_process
+
+    def distribute(self) -> None:
+        """Wrap model and optimiser for several processes (after resume loaded their state)."""
+        if self.accelerator is None:
+            return
+        world = self.accelerator.num_processes
+        smallest = len(self.train_idx) % self.batch_size or self.batch_size
+        if smallest < world:
+            raise ValueError(f"a batch of {smallest} frames cannot be shared by {world} processes; change batch_size")
+        self.forward, self.optimizer = self.accelerator.prepare(self.model, self.optimizer)
+
+    def any_process(self, flag: bool) -> bool:
+        """``flag`` of this process or of any other: every process must stop at the same step."""
+        if self.accelerator is None:
+            return flag
+        t = torch.tensor([float(flag)], device=self.device)
+        dist.all_reduce(t)
+        return bool(t.item())
 
     # -- RNG and resumption ---------------------------------------------------------------------------------
     def rng_state(self) -> dict[str, torch.Tensor]:
@@ -118,8 +159,12 @@ class _Run:
     def train_step(self, step: int) -> dict[str, float]:
         idx = self.batch_indices(step)
         targets, inputs = self.augmenter(self.data.take(idx, self.fields), self.generator)
-        terms = alignment_losses(self.model, self.model(inputs), targets, self.masks, self.cfg.loss)
-        bad = [name for name, value in terms.items() if not torch.isfinite(value)]
+        if self.accelerator is None:
+            terms = alignment_losses(self.model, self.model(inputs), targets, self.masks, self.cfg.loss)
+            loss, logged = terms["total"], terms
+        else:
+            loss, logged = self._shared_step(targets, inputs)
+        bad = [name for name, value in logged.items() if not torch.isfinite(value)]
         if bad:
             epoch = step // self.steps_per_epoch
             frames = idx.tolist()
@@ -127,9 +172,25 @@ class _Run:
                 f"non-finite loss ({', '.join(bad)}) at epoch {epoch}, step {step}; "
                 f"the batch's frame indices into the PairedTensors: {frames}", frames)
         self.optimizer.zero_grad(set_to_none=True)
-        terms["total"].backward()
+        self.accelerator.backward(loss) if self.accelerator else loss.backward()
         self.optimizer.step()
-        return {name: float(value.detach()) for name, value in terms.items()}
+        return {name: float(value.detach()) for name, value in logged.items()}
+
+    def _shared_step(self, targets: dict, inputs: dict) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+        """This process's loss on its rows of the global batch, and the terms averaged over all processes."""
+        world, rank = self.accelerator.num_processes, self.accelerator.process_index
+        sizes = [len(part) for part in torch.tensor_split(torch.arange(len(targets["glove"])), world)]
+        rows = slice(sum(sizes[:rank]), sum(sizes[: rank + 1]))
+        targets, inputs = ({k: v[rows] for k, v in d.items()} for d in (targets, inputs))
+        out = self.forward(inputs)
+        whole = out._replace(human=out.human._replace(z=_gather_rows(out.human.z, sizes, rank)),
+                             robot=out.robot._replace(z=_gather_rows(out.robot.z, sizes, rank)))
+        terms = alignment_losses(self.model, whole, targets, self.masks, self.cfg.loss)
+        loss = terms["total"] + (world - 1) * terms["contrastive"]
+        names = list(terms)
+        mean = torch.stack([terms[n].detach() for n in names]) * (sizes[rank] / sum(sizes))
+        dist.all_reduce(mean)
+        return loss, dict(zip(names, mean))
 
     @torch.no_grad()
     def validate(self) -> dict[str, float]:
@@ -169,7 +230,7 @@ def train(cfg: AlignConfig, data: PairedTensors, output_dir: str | Path, resume:
     if cfg.num_threads:
         torch.set_num_threads(cfg.num_threads)
     try:
-        return _loop(_Run(cfg, data), output_dir, root, resume)
+        return _loop(_Run(cfg, data, _accelerator()), output_dir, root, resume)
     finally:
         torch.set_num_threads(threads)
 
@@ -177,37 +238,57 @@ def train(cfg: AlignConfig, data: PairedTensors, output_dir: str | Path, resume:
 def _loop(run: _Run, output_dir: Path, root: Path, resume: bool) -> TrainResult:
     cfg = run.cfg
     step = run.resume(root / LAST) if resume else 0
+    run.distribute()
     total = cfg.epochs * run.steps_per_epoch
-    logger = _JsonLines(output_dir / LOG_NAME, keep_until_step=step)
+    logger = _JsonLines(output_dir / LOG_NAME, keep_until_step=step) if run.is_main else None
     saved_step = step if resume else None
 
     def save() -> None:
         nonlocal saved_step
         if saved_step != step:
-            save_checkpoint(root, step, run.model, cfg, run.data.meta, run.optimizer, run.rng_state(), run.info())
+            if run.is_main:
+                save_checkpoint(root, step, run.model, cfg, run.data.meta, run.optimizer, run.rng_state(), run.info())
+            if run.accelerator:
+                run.accelerator.wait_for_everyone()
             saved_step = step
 
+    def write(record: dict) -> None:
+        if logger:
+            logger.write(record)
+
     val_metrics: dict[str, float] = {}
-    with _deferred_interrupt() as interrupted, tqdm(total=total, initial=step, desc="align", unit="step") as bar:
+    with _deferred_interrupt() as interrupted, \
+            tqdm(total=total, initial=step, desc="align", unit="step", disable=not run.is_main) as bar:
         while step < total:
             terms = run.train_step(step)
             epoch = step // run.steps_per_epoch
             step += 1
-            logger.write({"split": "train", "epoch": epoch, "step": step, **terms})
+            write({"split": "train", "epoch": epoch, "step": step, **terms})
             bar.update()
             bar.set_postfix(loss=f"{terms['total']:.3f}", val_h2r_top1=f"{val_metrics.get('h2r_top1', float('nan')):.2f}")
             if step % run.steps_per_epoch == 0:
                 if (epoch + 1) % cfg.val_every == 0 or step == total:
                     val_metrics = run.validate()
-                    logger.write({"split": "val", "epoch": epoch, "step": step, **val_metrics})
+                    write({"split": "val", "epoch": epoch, "step": step, **val_metrics})
                 if (epoch + 1) % cfg.checkpoint_every == 0 or step == total:
                     save()
-            if interrupted():
+            if run.any_process(interrupted()):
                 save()
                 log.warning("interrupted at step %d; checkpoint saved, resume with resume=True", step)
                 raise KeyboardInterrupt
     val_metrics = val_metrics or run.validate()  # a resumed run that had already finished
     return TrainResult(run.model.eval(), step, val_metrics, root / LAST / MODEL_DIR)
+
+
+def _gather_rows(x: torch.Tensor, sizes: list[int], rank: int) -> torch.Tensor:
+    """Every process's rows of ``x`` in process order (``sizes`` known to all); only this process's own rows
+    carry gradient."""
+    padded = F.pad(x.detach(), (0, 0, 0, max(sizes) - len(x))).contiguous()
+    parts = [torch.empty_like(padded) for _ in sizes]
+    dist.all_gather(parts, padded)
+    parts = [part[:n] for part, n in zip(parts, sizes)]
+    parts[rank] = x
+    return torch.cat(parts)
 
 
 class _JsonLines:

@@ -18,8 +18,7 @@ IMAGE_SIZE = 64
 def env_features(env_type: str) -> dict:
     from lerobot.envs.configs import EnvConfig
 
-    if env_type not in EnvConfig.get_known_choices():
-        pytest.skip(f"env type {env_type!r} is not registered (lerobot_unitachand.sim.tasks)")
+    assert env_type in EnvConfig.get_known_choices(), f"env type {env_type!r} is not registered (lerobot_unitachand.sim.tasks)"
     return EnvConfig.get_choice_class(env_type)(image_size=IMAGE_SIZE).features
 
 

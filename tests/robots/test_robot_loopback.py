@@ -58,6 +58,10 @@ def _canfd(rig) -> int:
     return sum(m.get("command") == "movej_canfd" for _, m in rig.realman.received)
 
 
+def _state_queries(rig) -> int:
+    return sum(m.get("command") == "get_current_arm_state" for _, m in rig.realman.received)
+
+
 def _wait_arm_stopped(rig) -> None:
     wait_until(lambda: any(m.get("command") == "set_arm_stop" for _, m in rig.realman.received), what="set_arm_stop")
 
@@ -70,7 +74,12 @@ def test_teleop_grasps_the_simulated_ball(robot, teleop, rig):
     assert not open_.any() and grasp[FINGER_PADS].any() and not grasp[PALM].any()
     assert set(obs[-1]) == set(robot.observation_features)
     np.testing.assert_allclose([obs[-1][k] for k in names.arm_joints(6)], rig.realman.q, atol=1e-3)
-    assert _canfd(rig) > 0 and robot.arm.poller.value.source == "push"  # state from the UDP push, not queries
+    assert _canfd(rig) > 0
+    # state comes from the UDP push: the 100 Hz poller would send >= 2.5 queries per 40 Hz observation otherwise;
+    # a query only fills in when the push is late (a loaded machine), which must stay the exception
+    pushed = robot.arm.arm._pushed
+    assert pushed is not None and pushed.source == "push" and time.monotonic() - pushed.t < 1.0
+    assert _state_queries(rig) < len(obs)
 
 
 def test_sent_action_is_capped_per_tick(robot, rig):

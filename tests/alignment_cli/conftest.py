@@ -1,0 +1,49 @@
+"""Fixtures of the alignment CLI tests: one small model trained and evaluated through the CLI, reused."""
+
+import io
+import json
+from contextlib import redirect_stdout
+
+import pytest
+import torch
+
+from lerobot_unitachand.cli.main import main
+
+# A small, fast recipe for the 36-demonstration fixture: higher lr, small batches, 20 epochs (~220 steps).
+TINY = ["--epochs", "20", "--batch_size", "64", "--lr", "1e-3", "--num_threads", "1", "--val_every", "5",
+        "--checkpoint_every", "10"]
+
+
+@pytest.fixture(autouse=True)
+def _one_thread():
+    """Tiny models: one thread is as fast, and immune to OpenMP spin-waits on a busy machine."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
+
+
+def cli(*args) -> tuple[int, str]:
+    """Run ``unitachand ...`` in-process; (exit code, stdout)."""
+    out = io.StringIO()
+    with redirect_stdout(out):
+        code = main([str(a) for a in args])
+    return code, out.getvalue()
+
+
+@pytest.fixture(scope="session")
+def trained_run(paired_dataset, tmp_path_factory):
+    run = tmp_path_factory.mktemp("align_cli") / "run"
+    code, _ = cli("align", "train", "--dataset", paired_dataset, "--output_dir", run, *TINY)
+    assert code == 0
+    return run
+
+
+@pytest.fixture(scope="session")
+def evaluation(trained_run, paired_dataset, tmp_path_factory):
+    """(output folder, the --json report printed on stdout)."""
+    out = tmp_path_factory.mktemp("align_eval")
+    code, stdout = cli("align", "eval", trained_run, "--dataset", paired_dataset, "--out", out, "--json",
+                       "--tsne_frames", 300, "--num_threads", 1)
+    assert code == 0
+    return out, json.loads(stdout)
