@@ -15,3 +15,14 @@ def paired_dataset(tmp_path_factory):
     out = tmp_path_factory.mktemp("paired") / "paired36"
     assert main(["sim", "paired", "--trajectories", str(SMALL_PAIRED_TRAJECTORIES), "--seed", "7", "--out", str(out)]) == 0
     return out
+
+
+@pytest.fixture
+def one_torch_thread():
+    """Run a test on one torch thread (tiny models: as fast, and immune to OpenMP spin-waits), then restore."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)

@@ -22,9 +22,12 @@ def add_parser(subparsers) -> None:
 
 def add_size_options(p) -> None:
     p.add_argument("--full", action="store_true", help="paper-sized run (688 paired trajectories, 200 alignment epochs, ...)")
-    p.add_argument("--trials", type=int, default=None, help="evaluation episodes per cell (default: 8, --full: 20)")
-    p.add_argument("--seeds", type=int, default=None, help="training seeds per cell (default: 1, --full: 3)")
+    p.add_argument("--trials", type=int, default=None, help="evaluation episodes per cell (default and --full: 20)")
+    p.add_argument("--seeds", type=int, default=None, help="training seeds per cell (default 1)")
     p.add_argument("--workers", type=int, default=None, help="parallel jobs (default 2)")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override one size, e.g. paired_trajectories=200, align_epochs=100, steps=600 (every task) "
+                        "or steps.oneshot=400; repeatable")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
 
 
@@ -35,17 +38,24 @@ def sizes_from(args):
         value = getattr(args, name)
         if value is not None and value < 1:
             raise SystemExit(f"--{name} must be >= 1, got {value}")
-    return (FULL if args.full else REDUCED).with_(trials=args.trials, seeds=args.seeds, workers=args.workers)
+    sizes = (FULL if args.full else REDUCED).with_(trials=args.trials, seeds=args.seeds, workers=args.workers)
+    try:
+        return sizes.overridden(args.set)
+    except ValueError as error:
+        raise SystemExit(f"--set: {error}") from None
 
 
 def run_tables(out: Path, tables: str, sizes, as_json: bool) -> dict:
     from lerobot_unitachand.experiments import report
-    from lerobot_unitachand.experiments.runner import Runner
+    from lerobot_unitachand.experiments.runner import Runner, StageError
     from lerobot_unitachand.experiments.tables import cells
 
-    runner = Runner(out, sizes)
     start = time.perf_counter()
-    records = runner.run_cells(cells(tables))
+    try:
+        runner = Runner(out, sizes)
+        records = runner.run_cells(cells(tables))
+    except (StageError, ValueError) as error:
+        raise SystemExit(f"error: {error}") from None
     runner.timings["total"] = time.perf_counter() - start
     result = report.write(out, records, runner.timings, dataclasses.asdict(sizes))
     if as_json:

@@ -1,8 +1,9 @@
 """Results of an experiment run: success rates with 95 % intervals, beside the paper's numbers.
 
-A cell's rate pools its trials over training seeds. The interval is a two-level bootstrap (resample seeds,
-then trials within each seed; 2000 draws, percentiles 2.5 and 97.5), so it widens when seeds disagree; with
-one seed it is the ordinary bootstrap over trials.
+A cell's rate pools its trials over training seeds. The 95 % interval is the wider of two: the Wilson score
+interval of the pooled trials (never empty, also at 0/N or N/N, where a bootstrap collapses to a point) and a
+two-level bootstrap (resample seeds, then trials within each seed; 2000 draws, percentiles 2.5 and 97.5),
+which widens it when training seeds disagree.
 """
 
 import json
@@ -19,16 +20,24 @@ from lerobot_unitachand.experiments.tables import TABLES  # noqa: E402
 BOOTSTRAP = 2000
 
 
+def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion, as fractions."""
+    p = successes / n
+    centre, half = p + z * z / (2 * n), z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return max((centre - half) / (1 + z * z / n), 0.0), min((centre + half) / (1 + z * z / n), 1.0)
+
+
 def interval(per_seed: list[list[bool]], rng: np.random.Generator) -> tuple[float, float, float]:
     """(rate, low, high) in % from the successes of each seed."""
     seeds = [np.asarray(s, dtype=float) for s in per_seed if len(s)]
-    rate = 100 * float(np.concatenate(seeds).mean())
+    pooled = np.concatenate(seeds)
     draws = []
     for _ in range(BOOTSTRAP):
         picked = [seeds[i] for i in rng.integers(len(seeds), size=len(seeds))]
         draws.append(np.concatenate([s[rng.integers(len(s), size=len(s))] for s in picked]).mean())
-    low, high = np.percentile(draws, [2.5, 97.5]) * 100
-    return rate, float(low), float(high)
+    low, high = np.percentile(draws, [2.5, 97.5])
+    w_low, w_high = wilson(int(pooled.sum()), len(pooled))
+    return 100 * float(pooled.mean()), 100 * float(min(low, w_low)), 100 * float(max(high, w_high))
 
 
 def summarise(records: list[dict], seed: int = 0) -> list[dict]:

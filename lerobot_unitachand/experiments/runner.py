@@ -9,6 +9,7 @@ long-lived worker processes that call the tools' own ``main()`` with the job's c
 path as the console scripts, without paying LeRobot's ~5 s import for every one of dozens of jobs.
 """
 
+import dataclasses
 import json
 import logging
 import os
@@ -43,12 +44,19 @@ def _failure(tool: str, code, log_file: Path) -> StageError:
 
 
 def _run(args: list, log_file: Path) -> None:
-    """Run a tool as a subprocess, its output to ``log_file``; a failure raises with the log's tail."""
+    """Run a tool as a subprocess, its output (progress bars included) to the terminal and to ``log_file``;
+    a failure raises with the log's tail."""
     log_file.parent.mkdir(parents=True, exist_ok=True)
-    with open(log_file, "w") as out:
-        result = subprocess.run([str(a) for a in args], stdout=out, stderr=subprocess.STDOUT, env={**os.environ, **ENV})
-    if result.returncode != 0:
-        raise _failure(Path(str(args[0])).name, result.returncode, log_file)
+    args = [str(a) for a in args]
+    print(f"[experiment] {' '.join([Path(args[0]).name, *args[1:]])}  (log: {log_file})", file=sys.stderr, flush=True)
+    with open(log_file, "wb") as out, subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                                       env={**os.environ, **ENV}) as process:
+        while chunk := process.stdout.read1(4096):
+            out.write(chunk)
+            sys.stderr.buffer.write(chunk)
+            sys.stderr.flush()
+    if process.returncode != 0:
+        raise _failure(Path(args[0]).name, process.returncode, log_file)
 
 
 def _init_tool_worker() -> None:
@@ -91,6 +99,20 @@ class Runner:
         self.out, self.sizes = Path(out), sizes
         self.data, self.logs = self.out / "data", self.out / "logs"
         self.timings: dict[str, float] = {}
+        self._claim_folder()
+
+    def _claim_folder(self) -> None:
+        """Record the sizes in ``<out>/sizes.json``; refuse a folder cached with other sizes (it would mix runs)."""
+        mine = {k: v for k, v in dataclasses.asdict(self.sizes).items() if k != "workers"}
+        stamp = self.out / "sizes.json"
+        if stamp.exists():
+            theirs = json.loads(stamp.read_text())
+            changed = {k: (theirs.get(k), v) for k, v in mine.items() if theirs.get(k) != v}
+            if changed:
+                raise StageError(f"{self.out} holds a run with other sizes ({', '.join(f'{k}: {a} -> {b}' for k, (a, b) in changed.items())}); "
+                                 "use another --out, or delete the folder to start over")
+        self.out.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(json.dumps(mine, indent=2) + "\n")
 
     def _stage(self, name: str, fn):
         start = time.perf_counter()
@@ -112,6 +134,14 @@ class Runner:
                                                    "--epochs", s.align_epochs, "--batch_size", s.align_batch, "--lr", s.align_lr,
                                                    "--seed", s.seed], self.logs / "align.log"))
         return encoder
+
+    def alignment_diagnostics(self) -> Path:
+        """``unitachand align eval`` of the trained encoder on the paired validation split (tables + figures)."""
+        folder = self.out / "align" / "eval"
+        if not (folder / "diagnostics.json").exists():
+            self._stage("alignment diagnostics", lambda: _run([BIN / "unitachand", "align", "eval", self.out / "align", "--dataset",
+                                                               self.data / "paired", "--out", folder], self.logs / "align_eval.log"))
+        return folder
 
     def demos(self, task: str, domain: str, episodes: int) -> Path:
         path = self.data / f"{task}_{domain}_{episodes}"
@@ -160,6 +190,8 @@ class Runner:
                 "--policy.device=cpu", f"--save_freq={steps}", f"--log_freq={max(steps // 10, 1)}"]
         if encoder is not None:
             args.append(f"--policy.encoder_path={encoder}")
+        if cell.task == "oneshot":
+            args += [f"--policy.optimizer_lr={s.oneshot_lr}", f"--policy.optimizer_lr_backbone={s.oneshot_lr_backbone}"]
         return "lerobot-train", args, str(self.logs / "train" / f"{cell.table}_{run.name}.log")
 
     def _eval_dir(self, cell: Cell, seed: int, k: int) -> Path:
@@ -202,7 +234,10 @@ class Runner:
 
     def run_cells(self, cells: tuple[Cell, ...], progress: bool = True) -> list[dict]:
         """Train and evaluate every cell for every seed; returns one record per (cell, seed)."""
-        encoder = self.encoder() if any(needs_encoder(c) for c in cells) else None
+        encoder = None
+        if any(needs_encoder(c) for c in cells):
+            encoder = self.encoder()
+            self.alignment_diagnostics()
         data = {c.key: self.training_data(c) for c in cells}
         runs = [(c, seed) for c in cells for seed in range(self.sizes.seeds)]
         self._pool_run("policy training", [self.train_job(c, s, data[c.key], encoder if needs_encoder(c) else None) for c, s in runs], progress)

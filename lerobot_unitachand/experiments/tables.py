@@ -69,12 +69,13 @@ TABLES: dict[str, tuple[Cell, ...]] = {
 }
 
 
-def cells(table: str) -> tuple[Cell, ...]:
-    if table == "all":
-        return tuple(c for t in TABLES.values() for c in t)
-    if table not in TABLES:
-        raise ValueError(f"table: expected one of {[*TABLES, 'all']}, got {table!r}")
-    return TABLES[table]
+def cells(tables: str) -> tuple[Cell, ...]:
+    """The cells of ``tables``: one table name, several joined by commas, or ``all``."""
+    names = list(TABLES) if tables == "all" else tables.split(",")
+    unknown = [n for n in names if n not in TABLES]
+    if unknown or not names:
+        raise ValueError(f"tables: expected names among {[*TABLES, 'all']} (comma-separated), got {tables!r}")
+    return tuple(c for n in dict.fromkeys(names) for c in TABLES[n])
 
 
 def needs_encoder(cell: Cell) -> bool:

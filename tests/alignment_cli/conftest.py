@@ -5,7 +5,6 @@ import json
 from contextlib import redirect_stdout
 
 import pytest
-import torch
 
 from lerobot_unitachand.cli.main import main
 
@@ -15,12 +14,8 @@ TINY = ["--epochs", "20", "--batch_size", "64", "--lr", "1e-3", "--num_threads",
 
 
 @pytest.fixture(autouse=True)
-def _one_thread():
+def _one_thread(one_torch_thread):
     """Tiny models: one thread is as fast, and immune to OpenMP spin-waits on a busy machine."""
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(threads)
 
 
 def cli(*args) -> tuple[int, str]:
