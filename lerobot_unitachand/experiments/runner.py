@@ -94,6 +94,17 @@ def _tool_job(tool: str, args: list[str], log_file: str) -> str | None:
             os.dup2(saved[1], 2)
 
 
+def _produce(path: Path, make, keep_partial: bool = False) -> None:
+    """Make ``path`` through ``<path>.partial`` (``make(partial)`` runs the tool), renamed when complete, so a
+    crash or Ctrl-C never leaves a folder the cache would take for finished. ``keep_partial``: the tool resumes
+    an interrupted folder by itself (``sim paired``), so it is kept for the next run."""
+    partial = path.with_name(path.name + ".partial")
+    if partial.exists() and not keep_partial:
+        shutil.rmtree(partial)
+    make(partial)
+    partial.rename(path)
+
+
 class Runner:
     def __init__(self, out: Path, sizes: Sizes):
         self.out, self.sizes = Path(out), sizes
@@ -125,8 +136,9 @@ class Runner:
         """Paired data and the aligned encoders (``<out>/align/encoder``)."""
         s, paired, run = self.sizes, self.data / "paired", self.out / "align"
         if not paired.exists():
-            self._stage("paired data", lambda: _run([BIN / "unitachand", "sim", "paired", "--trajectories", s.paired_trajectories,
-                                                     "--seed", s.seed, "--workers", s.workers, "--out", paired], self.logs / "paired.log"))
+            self._stage("paired data", lambda: _produce(paired, lambda to: _run(
+                [BIN / "unitachand", "sim", "paired", "--trajectories", s.paired_trajectories, "--seed", s.seed,
+                 "--workers", s.workers, "--out", to], self.logs / "paired.log"), keep_partial=True))
         encoder = run / "encoder"
         if not (encoder / "model.safetensors").exists():
             shutil.rmtree(run, ignore_errors=True)
@@ -147,12 +159,13 @@ class Runner:
         path = self.data / f"{task}_{domain}_{episodes}"
         if not path.exists():
             args = [BIN / "unitachand", "demos", "--task", task, "--domain", domain, "--episodes", episodes,
-                    "--seed", self.sizes.seed + (0 if domain == "human" else 1), "--out", path]
+                    "--seed", self.sizes.seed + (0 if domain == "human" else 1), "--repo-id", f"local/{path.name}"]
             if task == "oneshot":
                 args += ["--image-size", self.sizes.image_size]
             if task == "softhard":
                 args += ["--objects", "seen"]  # the paper's human demonstrations use the seen objects
-            self._stage("demonstrations", lambda: _run(args, self.logs / f"demos_{path.name}.log"))
+            self._stage("demonstrations", lambda: _produce(path, lambda to: _run([*args, "--out", to],
+                                                                                 self.logs / f"demos_{path.name}.log")))
         return path
 
     def training_data(self, cell: Cell) -> Path:
@@ -165,9 +178,9 @@ class Runner:
         human = self.demos(cell.task, "human", s.demos[cell.task])
         mixed = self.data / f"{cell.task}_mixed"
         if not mixed.exists():
-            self._stage("co-training mix", lambda: _run([BIN / "unitachand", "dataset", "mix", "--human", human, "--robot", robot,
-                                                        "--robot-episodes", s.robot_demos, "--robot-weight", s.robot_weight,
-                                                        "--out", mixed], self.logs / "mix.log"))
+            self._stage("co-training mix", lambda: _produce(mixed, lambda to: _run(
+                [BIN / "unitachand", "dataset", "mix", "--human", human, "--robot", robot, "--robot-episodes", s.robot_demos,
+                 "--robot-weight", s.robot_weight, "--repo-id", f"local/{mixed.name}", "--out", to], self.logs / "mix.log")))
         return mixed
 
     # -- policies ---------------------------------------------------------------------------------------

@@ -60,11 +60,13 @@ REDUCED = Sizes(
     oneshot_lr=3e-4, oneshot_lr_backbone=1e-4, trials=20, seeds=1,
 )
 
-# the paper's data and alignment sizes (688 paired trajectories, 200 epochs, batch 1024, lr 5e-5) and policy
-# batches (implementation table); policy steps sized so that `experiment all --full` takes about an hour per
-# training seed on 2 cores (LeRobot's per-sample loading, ~2-30 ms, and the ResNet-18 bound it), 20 trials
+# the paper's data sizes (688 paired trajectories) and policy batches (implementation table); alignment at
+# 100 epochs, batch 256, lr 1e-3 (the paper's recipe, 200 epochs at batch 1024 and lr 5e-5, is the default
+# of `unitachand align train` but reaches only a third of this retrieval on our simulator); policy steps
+# sized so that `experiment all --full` takes about an hour per training seed on 2 cores (LeRobot's
+# per-sample loading, ~2-30 ms, and the ResNet-18 bound it), 20 trials
 FULL = Sizes(
-    paired_trajectories=688, align_epochs=200, align_batch=1024, align_lr=5e-5,
+    paired_trajectories=688, align_epochs=100, align_batch=256, align_lr=1e-3,
     demos={"softhard": 40, "locating": 60, "compliant": 50, "classification": 100, "oneshot": 40},
     robot_demos=1, robot_weight=20,
     steps={"softhard": 1500, "locating": 400, "compliant": 2000, "classification": 2000, "oneshot": 800},

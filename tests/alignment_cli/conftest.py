@@ -1,29 +1,15 @@
 """Fixtures of the alignment CLI tests: one small model trained and evaluated through the CLI, reused."""
 
-import io
 import json
-from contextlib import redirect_stdout
 
 import pytest
 
-from lerobot_unitachand.cli.main import main
-
-# A small, fast recipe for the 36-demonstration fixture: higher lr, small batches, 20 epochs (~220 steps).
-TINY = ["--epochs", "20", "--batch_size", "64", "--lr", "1e-3", "--num_threads", "1", "--val_every", "5",
-        "--checkpoint_every", "10"]
+from align_cli import TINY, cli
 
 
 @pytest.fixture(autouse=True)
 def _one_thread(one_torch_thread):
     """Tiny models: one thread is as fast, and immune to OpenMP spin-waits on a busy machine."""
-
-
-def cli(*args) -> tuple[int, str]:
-    """Run ``unitachand ...`` in-process; (exit code, stdout)."""
-    out = io.StringIO()
-    with redirect_stdout(out):
-        code = main([str(a) for a in args])
-    return code, out.getvalue()
 
 
 @pytest.fixture(scope="session")

@@ -1,6 +1,6 @@
 import json
 
-from conftest import cli
+from align_cli import cli
 from test_train_eval import assert_png
 
 TINY = ["--epochs", "1", "--batch_size", "64", "--lr", "1e-3", "--num_threads", "1"]

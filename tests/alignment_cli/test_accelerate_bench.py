@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from safetensors.torch import load_file
 
-from conftest import cli
+from align_cli import cli
 
 BIN = Path(sys.executable).parent
 RECIPE = ["--epochs", "1", "--batch_size", "64", "--num_threads", "1"]

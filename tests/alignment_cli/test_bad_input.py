@@ -6,7 +6,7 @@ import shutil
 import pytest
 
 import lerobot_unitachand.alignment.train as train_module
-from conftest import cli
+from align_cli import cli
 
 
 def _broken_copy(src, dst, edit):

@@ -5,7 +5,7 @@ import signal
 from safetensors.torch import load_file
 
 import lerobot_unitachand.alignment.train as train_module
-from conftest import cli
+from align_cli import cli
 
 RECIPE = ["--epochs", "2", "--batch_size", "64", "--num_threads", "1"]  # 11 steps per epoch on the fixture
 

@@ -50,7 +50,8 @@ def _kill_when_ready(mode, tmp_path, sig):
     """Run the child in ``mode`` until it has handled two episodes, then send ``sig``; return the paths."""
     paths = {name: tmp_path / name for name in ("stage", "ds", "ready")}
     child = subprocess.Popen([sys.executable, str(CHILD), mode, *(str(paths[n]) for n in ("stage", "ds", "ready"))],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # a background shell ignores SIGINT
     return child, paths, sig
 
 

@@ -11,6 +11,7 @@ from lerobot_unitachand.drivers.errors import DeviceConnectionError, DeviceError
 from lerobot_unitachand.drivers.realman import RealManArm
 from lerobot_unitachand.emulators.realman_server import RealManEmulator, joints_from_wire
 from lerobot_unitachand.kinematics.realman import arm_model
+from lerobot_robot_unitachand.loopback import push_port  # one push port per process: the SDK hears only ~5
 
 HANDSHAKE = ["get_arm_software_info", "get_arm_current_trajectory", "get_realtime_push", "get_current_work_frame",
              "get_current_tool_frame", "get_install_pose", "get_joint_min_pos", "get_joint_max_pos",
@@ -20,7 +21,7 @@ Q = np.array([0.3, -0.2, 0.5, 0.1, 0.4, -0.3])
 
 @pytest.fixture
 def controller():
-    emulator = RealManEmulator(push_port=free_port()).start()
+    emulator = RealManEmulator(push_port=push_port()).start()
     yield emulator
     emulator.stop()
 
@@ -147,7 +148,7 @@ def test_servo_reconnects_after_the_controller_restarts(arm, controller):
 
 
 def test_rm75(controller):
-    with RealManEmulator(model="RM75", push_port=free_port()) as rm75:
+    with RealManEmulator(model="RM75", push_port=push_port()) as rm75:
         with RealManArm(*rm75.address, model="RM75") as arm:
             q = np.linspace(-0.3, 0.3, 7)
             arm.move_joints(q, speed=1.0)

@@ -125,7 +125,8 @@ def test_paired_dataset_is_a_lerobot_dataset_with_our_meta(paired_dataset):
 def test_interrupted_generation_resumes_and_never_looks_complete(tmp_path):
     out = tmp_path / "paired"
     cmd = [sys.executable, "-m", "lerobot_unitachand.cli.main", "sim", "paired", "--trajectories", "12", "--seed", "2", "--out", str(out)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # even if ours is ignored
     stage = tmp_path / "paired.stage"
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline and len(list(stage.glob("episode_*"))) < 3:
