@@ -1,21 +1,4 @@
 """Helpers shared by the driver tests (a uniquely named module: conftest.py is not importable by name)."""
 
-import socket
-import time
-
-
-def wait_until(predicate, timeout: float = 5.0, what: str = "condition"):
-    """Poll ``predicate`` until it is truthy (a wait, not a timing assertion)."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"{what} not reached within {timeout} s")
-
-
-def free_port(kind=socket.SOCK_STREAM) -> int:
-    with socket.socket(socket.AF_INET, kind) as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
+from lerobot_robot_unitachand.loopback import free_port  # noqa: F401 - re-exported for the tests
+from polling import wait_until  # noqa: F401 - re-exported for the tests

@@ -4,21 +4,10 @@
 """
 
 import subprocess
-import time
 
 from lerobot_robot_unitachand import RealManInspireConfig, UnitachandGloveConfig
 from lerobot_robot_unitachand.loopback import Loopback
-
-
-def wait_until(predicate, timeout: float = 5.0, what: str = "condition"):
-    """Poll ``predicate`` until it is truthy (a wait, not a timing assertion)."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"{what} not reached within {timeout} s")
+from polling import wait_until  # noqa: F401 - re-exported for the tests
 
 
 class Rig(Loopback):
